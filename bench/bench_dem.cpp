@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
   double warmup_s = 0.0;
   double coord = 0.0, mem_per = 0.0, pairs_per = 0.0;
   std::size_t n = 0;
-  long rebuilds = 0;
+  long rebuilds = 0, near_builds = 0;
+  double near_per = 0.0;
   for (int r = 0; r < reps; ++r) {
     const cases::Case c = cases::load_case(scene_file, sets);
     cases::Scene sc = cases::build_scene(c);
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
     const auto tw = std::chrono::steady_clock::now();
     sim.run(warmup);
     warmup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
-    const long rb0 = sim.rebuild_count();
+    const long rb0 = sim.rebuild_count(), nb0 = sim.near_build_count();
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -67,13 +68,16 @@ int main(int argc, char** argv) {
     pairs_per = double(sim.neighbors().size()) / n;
     mem_per = double(sim.memory_bytes() + sim.bodies().memory_bytes()) / n;
     rebuilds = sim.rebuild_count() - rb0;
+    near_builds = sim.near_build_count() - nb0;
+    near_per = double(sim.near_size()) / n;
   }
   std::sort(rates.begin(), rates.end());
   const double med = rates[rates.size() / 2];
   std::sort(clump_rates.begin(), clump_rates.end());
   std::printf("powderbed scene=%s N=%zu threads=%d steps=%d reps=%d rebuilds=%ld coordination=%.3f "
-              "pairs/particle=%.2f state_bytes/particle=%.0f peak_rss_delta_bytes/particle=%.0f\n",
-              scene_file.c_str(), n, threads, steps, reps, rebuilds, coord, pairs_per, mem_per,
+              "pairs/particle=%.2f near_builds=%ld near/particle=%.2f state_bytes/particle=%.0f "
+              "peak_rss_delta_bytes/particle=%.0f\n",
+              scene_file.c_str(), n, threads, steps, reps, rebuilds, coord, pairs_per, near_builds, near_per, mem_per,
               1024.0 * double(peak_rss_kib() - rss0) / std::max<std::size_t>(n, 1));
   std::printf("particle-steps/s: %.4g\n", med);
   if (n_clumps > 0) {

@@ -138,11 +138,13 @@ void Simulation::half_kick_and_drift() {
   const Vec3* f = p_.f.data();
   const Vec3* t = p_.torque.data();
   const Vec3* x0 = x_at_build_.data();
+  const Vec3* xn = x_at_near_.data();
+  const double lim2_near = 0.25 * near_skin_ * near_skin_;
   const double* inv_mass = p_.inv_mass.data();
   const double* inv_inertia = p_.inv_inertia.data();
   const int* body = p_.body.data();
-  bool bad = false, moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : bad, moved)
+  bool bad = false, moved = false, near_moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : bad, moved, near_moved)
   for (int i = 0; i < n; ++i) {
     if (body[i] < 0) {
       v[i] += (h * inv_mass[i]) * f[i];
@@ -152,9 +154,11 @@ void Simulation::half_kick_and_drift() {
     const double d2 = norm2(x[i] - x0[i]);
     bad = bad || !std::isfinite(d2);
     moved = moved || d2 > lim2;
+    near_moved = near_moved || norm2(x[i] - xn[i]) > lim2_near;
   }
   if (bad) non_finite_ = true;
   moved_ = moved;
+  near_moved_ = near_moved;
 }
 
 bool Simulation::needs_rebuild() const {
@@ -188,6 +192,7 @@ void Simulation::step() {
   ++step_;
   if (non_finite_) fail_non_finite();
   if (needs_rebuild()) rebuild();
+  else if (near_moved_) build_near(true);
   (this->*forces_)();
   (this->*gather_)(true);
   if (!bodies_.empty()) bodies_.gather_and_kick(p_, settings_.gravity, settings_.dt, true);
@@ -213,12 +218,12 @@ void Simulation::compute_forces() {
   Vec3* f_home = p_.f.data();       // the home side's sum; the gather adds the rest
   Vec3* t_home = p_.torque.data();
   const int* start = nl_.start.data();
-  const int* other = nl_.other.data();
+  const int* near_end = near_end_.data();
+  const NearEntry* near = near_.data();
   const ContactCoefficients* coef = pair_coef_.data();
-  PairForce* out = pair_out_.data();
+  PairState* state = pair_state_.data();
   PairReverse* rev = pair_rev_.data();
   const int* slot = pair_rev_slot_.data();
-  Vec3* hist = pair_hist_.data();
   const int* ws = wall_start_.data();
   const int* wid = wall_id_.data();
   const ContactCoefficients* wcoef = wall_coef_.data();
@@ -253,10 +258,9 @@ void Simulation::compute_forces() {
       max_ratio = std::max(max_ratio, batch_contacts<Tangential>(b, m, dt));
       for (int k = 0; k < m; ++k) {
         const int p = b.pair[k], i = b.home[k];
-        out[p] = PairForce{{b.fx[k], b.fy[k], b.fz[k]}, {b.gx[k], b.gy[k], b.gz[k]}, b.xi[k]};
+        state[p] = PairState{kHist ? Vec3{b.sx[k], b.sy[k], b.sz[k]} : Vec3{}, b.xi[k]};
         rev[slot[p]] = PairReverse{{-b.fx[k], -b.fy[k], -b.fz[k]},
                                    kHist ? b.laj[k] * Vec3{b.gx[k], b.gy[k], b.gz[k]} : Vec3{}};
-        if constexpr (kHist) hist[p] = Vec3{b.sx[k], b.sy[k], b.sz[k]};
         f_home[i] += Vec3{b.fx[k], b.fy[k], b.fz[k]};
         if constexpr (kHist) t_home[i] += b.la[k] * Vec3{b.gx[k], b.gy[k], b.gz[k]};
       }
@@ -292,17 +296,16 @@ void Simulation::compute_forces() {
       // advances) only when touching; about half the entries touch, so a
       // branch on it would be mispredicted half the time (measured: staging
       // only the geometry and gathering the rest for the kept entries is slower).
-      for (int p = start[i]; p < start[i + 1]; ++p) {
-        const int j = other[p];
+      for (int e = start[i]; e < near_end[i]; ++e) {
+        const int p = near[e].p, j = near[e].j;
         const Vec3 d = x[j] - xi_;
         const double dist2 = norm2(d), sum_r = ri + r[j];
         const bool touch = dist2 < sum_r * sum_r;
-        const bool ended = out[p].xi != 0.0;  // loaded always: no branch on touch
-        if (ended & !touch) {
+        const PairState ps = state[p];  // loaded always: no branch on touch
+        if ((ps.xi != 0.0) & !touch) {
           // Apart: clear what the contact left (rare: only when it just ended).
-          out[p] = PairForce{};
+          state[p] = PairState{};
           rev[slot[p]] = PairReverse{};
-          if constexpr (kHist) hist[p] = Vec3{};
         }
         b.pair[m] = p; b.home[m] = i;
         b.dx[m] = d.x; b.dy[m] = d.y; b.dz[m] = d.z; b.d2[m] = dist2; b.sum_r[m] = sum_r;
@@ -313,8 +316,7 @@ void Simulation::compute_forces() {
         b.wjx[m] = wj.x; b.wjy[m] = wj.y; b.wjz[m] = wj.z;
         const ContactCoefficients& cf = coef[p];
         b.rho[m] = cf.rho; b.c_n[m] = cf.c_n; b.kt_r[m] = cf.kt_r; b.at_r[m] = cf.at_r; b.mu[m] = cf.mu;
-        if constexpr (kHist) { b.sx[m] = hist[p].x; b.sy[m] = hist[p].y; b.sz[m] = hist[p].z; }
-        else { b.sx[m] = 0.0; b.sy[m] = 0.0; b.sz[m] = 0.0; }
+        b.sx[m] = ps.s.x; b.sy[m] = ps.s.y; b.sz[m] = ps.s.z;
         m += touch;
         if (m == PairBatch::kSize) { flush(m); m = 0; }
       }
@@ -443,10 +445,10 @@ void Simulation::rebuild() {
   // Keep the history of touching pairs under persistent keys.
   HistoryMap pair_map, wall_map;
   if (history_) {
-    if (!pair_hist_.empty())
+    if (!pair_state_.empty())
       for (std::size_t i = 0; i < n; ++i)
         for (int q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
-          if (norm2(pair_hist_[q]) > 0.0) pair_map.add(p_.id[i], p_.id[nl_.other[q]], pair_hist_[q]);
+          if (norm2(pair_state_[q].s) > 0.0) pair_map.add(p_.id[i], p_.id[nl_.other[q]], pair_state_[q].s);
     if (!wall_hist_.empty())
       for (std::size_t i = 0; i < n; ++i)
         for (int c = wall_start_[i]; c < wall_start_[i + 1]; ++c)
@@ -460,11 +462,10 @@ void Simulation::rebuild() {
   nl_.build(p_.x, p_.radius, p_.body, settings_.skin);
   const std::size_t np = nl_.size();
   pair_coef_.resize(np);
-  pair_out_.assign(np, PairForce{});
+  pair_state_.assign(np, PairState{});
   pair_rev_.assign(np, PairReverse{});
   pair_rev_slot_.resize(np);
   for (std::size_t q = 0; q < np; ++q) pair_rev_slot_[nl_.rev_pair[q]] = static_cast<int>(q);
-  if (history_) pair_hist_.assign(np, Vec3{});
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     for (int q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
@@ -472,7 +473,16 @@ void Simulation::rebuild() {
       const double r_eff = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
       const double m_eff = p_.contact_mass[i] * p_.contact_mass[j] / (p_.contact_mass[i] + p_.contact_mass[j]);
       pair_coef_[q] = PairTable::coefficients(pairs_(p_.material[i], p_.material[j]), r_eff, m_eff);
-      if (history_ && pair_map.size()) pair_hist_[q] = pair_map.find(p_.id[i], p_.id[j]);
+      if (history_ && pair_map.size()) {
+        pair_state_[q].s = pair_map.find(p_.id[i], p_.id[j]);
+        // The overlap now (-1 if apart), so the force loop clears the history
+        // of a pair that separated in this very step (not left stale until it
+        // touches again).
+        if (norm2(pair_state_[q].s) > 0.0) {
+          const double ov = p_.radius[i] + p_.radius[j] - std::sqrt(norm2(p_.x[j] - p_.x[i]));
+          pair_state_[q].xi = ov > 0.0 ? ov : -1.0;
+        }
+      }
     }
   }
   // Wall candidates within r + skin.
@@ -490,7 +500,16 @@ void Simulation::rebuild() {
     for (int c = wall_start_[i]; c < wall_start_[i + 1]; ++c) {
       wall_coef_[c] = PairTable::coefficients(pairs_(p_.material[i], walls_[wall_id_[c]].material),
                                               p_.radius[i], p_.contact_mass[i]);
-      if (history_ && wall_map.size()) wall_hist_[c] = wall_map.find_exact(p_.id[i], wall_id_[c]);
+      if (history_ && wall_map.size()) {
+        wall_hist_[c] = wall_map.find_exact(p_.id[i], wall_id_[c]);
+        // As for pairs: the overlap now, so a contact that ended in this very
+        // step has its history cleared by the force loop.
+        const PlaneWall& wl = walls_[wall_id_[c]];
+        if (norm2(wall_hist_[c]) > 0.0) {
+          const double ov = p_.radius[i] - dot(p_.x[i] - wl.point_at(time_), wl.normal);
+          wall_out_[c].xi = ov > 0.0 ? ov : -1.0;
+        }
+      }
     }
   if (!meshes_.empty()) rebuild_mesh_candidates();
   else mesh_start_.assign(n + 1, 0);
@@ -500,6 +519,53 @@ void Simulation::rebuild() {
   for (std::size_t k = 0; k < walls_.size(); ++k) wall_point_at_build_[k] = walls_[k].point_at(time_);
   if (!sphere_mat_.empty()) refresh_coefficients();
   ++rebuilds_;
+  build_near(false);
+}
+
+std::size_t Simulation::near_size() const {
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < near_end_.size(); ++i) c += near_end_[i] - nl_.start[i];
+  return c;
+}
+
+void Simulation::build_near(bool expired) {
+  // Adapt the near skin to how long the last near list lasted: a list
+  // rebuilt every few steps costs more than it saves, one that lasts long
+  // can be thinner. The choice never changes the forces.
+  const double skin = settings_.skin;
+  if (!settings_.near_list) near_skin_ = std::numeric_limits<double>::infinity();  // every entry, never expires
+  else if (near_skin_ <= 0.0 || near_skin_ > skin) near_skin_ = 0.25 * skin;
+  if (expired && settings_.near_list) {
+    const std::int64_t lasted = step_ - near_step_;
+    if (lasted < 8) near_skin_ = std::min(skin, 2.0 * near_skin_);
+    else if (lasted > 64) near_skin_ = std::max(0.125 * skin, 0.5 * near_skin_);
+  }
+  const int n = static_cast<int>(p_.size());
+  near_.resize(nl_.other.size());
+  near_end_.resize(n);
+  const Vec3* x = p_.x.data();
+  const double* r = p_.radius.data();
+  const double ns = near_skin_;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int e = nl_.start[i];
+    for (int p = nl_.start[i]; p < nl_.start[i + 1]; ++p) {
+      const int j = nl_.other[p];
+      const double reach = r[i] + r[j] + ns;
+      if (norm2(x[j] - x[i]) < reach * reach) {
+        near_[e++] = NearEntry{p, j};
+      } else if (pair_state_[p].xi != 0.0 || norm2(pair_state_[p].s) > 0.0) {
+        // Apart and left out until the next build: clear what it kept now.
+        pair_state_[p] = PairState{};
+        pair_rev_[pair_rev_slot_[p]] = PairReverse{};
+      }
+    }
+    near_end_[i] = e;
+  }
+  x_at_near_ = p_.x;
+  near_step_ = step_;
+  ++near_builds_;
+  near_moved_ = false;
 }
 
 void Simulation::rebuild_mesh_candidates() {
@@ -609,7 +675,7 @@ void Simulation::check_guards() {
   for (std::size_t i = 0; i < p_.size(); ++i) {
     for (int q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
       const int j = nl_.other[q];
-      const double ratio = pair_out_[q].xi / std::min(p_.radius[i], p_.radius[j]);
+      const double ratio = pair_state_[q].xi / std::min(p_.radius[i], p_.radius[j]);
       if (ratio > worst) { worst = ratio; wi = int(i); wj = j; }
     }
     for (int c = wall_start_[i]; c < wall_start_[i + 1]; ++c) {
@@ -659,7 +725,7 @@ double Simulation::kinetic_energy() const {
 
 std::size_t Simulation::contact_count() const {
   std::size_t c = 0;
-  for (const auto& o : pair_out_) c += o.xi > 0.0;
+  for (const auto& o : pair_state_) c += o.xi > 0.0;
   return c;
 }
 
@@ -709,7 +775,8 @@ std::vector<Simulation::Contact> Simulation::contacts() const {
   std::vector<Contact> out;
   for (std::size_t i = 0; i < p_.size(); ++i)
     for (int q = nl_.start[i]; q < nl_.start[i + 1]; ++q)
-      if (pair_out_[q].xi > 0.0) out.push_back({int(i), nl_.other[q], pair_out_[q].xi, pair_out_[q].f});
+      if (pair_state_[q].xi > 0.0)
+        out.push_back({int(i), nl_.other[q], pair_state_[q].xi, -pair_rev_[pair_rev_slot_[q]].f});
   return out;
 }
 
@@ -799,8 +866,9 @@ std::size_t Simulation::memory_bytes() const {
   std::size_t b = n * (5 * sizeof(Vec3) + 5 * sizeof(double) + 2 * sizeof(int) + sizeof(std::int64_t));
   b += x_at_build_.capacity() * sizeof(Vec3);
   b += (nl_.start.capacity() + nl_.other.capacity() + nl_.rev_start.capacity() + nl_.rev_pair.capacity()) * sizeof(int);
-  b += pair_coef_.capacity() * sizeof(ContactCoefficients) + pair_hist_.capacity() * sizeof(Vec3) +
-       pair_out_.capacity() * sizeof(PairForce) + pair_rev_.capacity() * sizeof(PairReverse) +
+  b += pair_coef_.capacity() * sizeof(ContactCoefficients) + pair_state_.capacity() * sizeof(PairState) +
+       pair_rev_.capacity() * sizeof(PairReverse) + near_.capacity() * sizeof(NearEntry) +
+       near_end_.capacity() * sizeof(int) + x_at_near_.capacity() * sizeof(Vec3) +
        pair_rev_slot_.capacity() * sizeof(int);
   b += wall_coef_.capacity() * sizeof(ContactCoefficients) + wall_hist_.capacity() * sizeof(Vec3) +
        wall_out_.capacity() * sizeof(PairForce) + (wall_start_.capacity() + wall_id_.capacity()) * sizeof(int);

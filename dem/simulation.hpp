@@ -31,6 +31,7 @@ struct SimulationSettings {
   std::string tangential = "history";  // "history" or "none"
   double max_overlap_ratio = 0.1;   // stop when xi / r_min exceeds this
   int sort_every = 50;              // re-sort spheres for locality every N rebuilds (0: never)
+  bool near_list = true;            // skip pairs known to be apart (same forces; false: visit every pair)
   double dt_bound = 0.0;            // the stability bound, reported in guard messages
 };
 
@@ -87,6 +88,9 @@ class Simulation {
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
   std::int64_t rebuild_count() const { return rebuilds_; }
+  std::int64_t near_build_count() const { return near_builds_; }
+  // Entries in the current near list (the pairs the force loop visits).
+  std::size_t near_size() const;
   double max_overlap_ratio() const { return max_overlap_ratio_; }  // of the last evaluation
   double peak_overlap_ratio() const { return peak_overlap_ratio_; }  // over the run
 
@@ -156,8 +160,15 @@ class Simulation {
 
   NeighborList nl_;
   std::vector<ContactCoefficients> pair_coef_;
-  std::vector<Vec3> pair_hist_;
-  std::vector<PairForce> pair_out_;
+  // What a pair entry keeps from step to step, in one 32-byte record: the
+  // tangential history s and the overlap xi (<= 0 when apart). The force loop
+  // streams this and the coefficients for every list entry, so the record is
+  // kept small; the pair's force is in its reverse share (-f).
+  struct alignas(32) PairState {
+    Vec3 s;
+    double xi = 0.0;
+  };
+  std::vector<PairState> pair_state_;
   // The other side's share of each pair, written by the force loop into the
   // reverse list's order (slot of entry p: pair_rev_slot_[p]) so the gather
   // reads it sequentially: force -f and torque (r_j - xi/2) n x F_t.
@@ -198,6 +209,21 @@ class Simulation {
 
   std::vector<Vec3> x_at_build_;
   double time_at_build_ = 0.0;
+  // The near list: the entries of the neighbor list whose gap was below
+  // near_skin_ when it was built, per sphere from nl_.start[i] to near_end_[i].
+  // Valid while no sphere has moved near_skin_/2 since (x_at_near_); every
+  // other entry is apart until then, so the force loop skips it and the
+  // forces are bitwise the same as over the whole list. near_skin_ adapts to
+  // how long the lists last (docs/architecture.md).
+  struct NearEntry { int p, j; };
+  std::vector<NearEntry> near_;
+  std::vector<int> near_end_;
+  std::vector<Vec3> x_at_near_;
+  double near_skin_ = 0.0;
+  std::int64_t near_step_ = 0;  // the step it was built at
+  std::int64_t near_builds_ = 0;
+  bool near_moved_ = false;
+  void build_near(bool expired);  // expired: the last one ran out (else a full rebuild)
   bool restoring_ = false;  // load_state: rebuild without re-sorting
   std::vector<Vec3> wall_point_at_build_;
   bool history_ = true;

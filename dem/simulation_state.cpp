@@ -24,7 +24,8 @@ namespace {
 // Version 2 adds the bodies' storage slots (RigidBodies::body_); version 1
 // files (identity slots) are still read.
 constexpr char kMagic1[8] = {'P', 'B', 'S', 'T', 'A', 'T', 'E', '1'};
-constexpr char kMagic[8] = {'P', 'B', 'S', 'T', 'A', 'T', 'E', '2'};
+constexpr char kMagic2[8] = {'P', 'B', 'S', 'T', 'A', 'T', 'E', '2'};
+constexpr char kMagic[8] = {'P', 'B', 'S', 'T', 'A', 'T', 'E', '3'};
 
 using binary::put;
 using binary::put_vec;
@@ -118,7 +119,11 @@ void Simulation::save_state(std::ostream& o) const {
   put_vec(o, p_.contact_mass); put_vec(o, p_.material); put_vec(o, p_.body); put_vec(o, p_.id);
   put_vec(o, x_at_build_);
   put<std::uint64_t>(o, hash_ints(nl_.other));
-  put_vec(o, pair_hist_); put_vec(o, pair_out_);
+  // v3: the pair records (history, overlap) and each pair's force on its home
+  // sphere (for the contact output of a resumed run; the next step recomputes it).
+  std::vector<Vec3> pair_f(pair_state_.size());
+  for (std::size_t q = 0; q < pair_f.size(); ++q) pair_f[q] = -pair_rev_[pair_rev_slot_[q]].f;
+  put_vec(o, pair_state_); put_vec(o, pair_f);
   put_vec(o, wall_id_); put_vec(o, wall_hist_); put_vec(o, wall_out_);
   put_vec(o, mesh_cand_);
   bodies_.save_state(o);
@@ -129,7 +134,8 @@ void Simulation::load_state(std::istream& in) {
   char magic[sizeof kMagic];
   in.read(magic, sizeof magic);
   const bool v1 = in && std::memcmp(magic, kMagic1, sizeof kMagic1) == 0;
-  if (!in || (!v1 && std::memcmp(magic, kMagic, sizeof kMagic) != 0))
+  const bool v2 = in && std::memcmp(magic, kMagic2, sizeof kMagic2) == 0;
+  if (!in || (!v1 && !v2 && std::memcmp(magic, kMagic, sizeof kMagic) != 0))
     throw std::runtime_error("checkpoint: not a powderbed state file (bad magic)");
   const double t = get<double>(in);
   const auto step = get<std::int64_t>(in);
@@ -145,11 +151,24 @@ void Simulation::load_state(std::istream& in) {
   std::vector<Vec3> x_build;
   get_vec(in, x_build);
   const auto nl_hash = get<std::uint64_t>(in);
-  std::vector<Vec3> pair_hist, wall_hist;
-  std::vector<PairForce> pair_out, wall_out;
+  std::vector<PairState> pair_state;
+  std::vector<Vec3> pair_f, wall_hist;
+  std::vector<PairForce> wall_out;
   std::vector<int> wall_id;
   std::vector<MeshCandidate> mesh_cand;
-  get_vec(in, pair_hist); get_vec(in, pair_out);
+  if (v1 || v2) {  // separate history and (force, torque direction, overlap) per pair
+    std::vector<Vec3> pair_hist;
+    std::vector<PairForce> pair_out;
+    get_vec(in, pair_hist); get_vec(in, pair_out);
+    pair_state.resize(pair_out.size());
+    pair_f.resize(pair_out.size());
+    for (std::size_t q = 0; q < pair_out.size(); ++q) {
+      pair_state[q] = PairState{q < pair_hist.size() ? pair_hist[q] : Vec3{}, pair_out[q].xi};
+      pair_f[q] = pair_out[q].f;
+    }
+  } else {
+    get_vec(in, pair_state); get_vec(in, pair_f);
+  }
   get_vec(in, wall_id); get_vec(in, wall_hist); get_vec(in, wall_out);
   get_vec(in, mesh_cand);
   bodies_.load_state(in, !v1);
@@ -158,16 +177,20 @@ void Simulation::load_state(std::istream& in) {
   const std::vector<Vec3> x_now = p_.x;
   p_.x = x_build;
   time_ = t_build;
-  pair_hist_.clear(); wall_hist_.clear(); mesh_cand_.clear(); mesh_start_.clear();
+  pair_state_.clear(); wall_hist_.clear(); mesh_cand_.clear(); mesh_start_.clear();
   restoring_ = true;
   rebuild();
   restoring_ = false;
-  if (hash_ints(nl_.other) != nl_hash || pair_out.size() != pair_out_.size() || wall_id != wall_id_ ||
+  if (hash_ints(nl_.other) != nl_hash || pair_state.size() != pair_state_.size() ||
+      pair_f.size() != pair_state_.size() || wall_id != wall_id_ ||
       mesh_cand.size() != mesh_cand_.size())
     throw std::runtime_error("checkpoint: the rebuilt contact lists differ from the saved ones "
                              "(was the state saved from a different case?)");
-  if (history_) { pair_hist_ = std::move(pair_hist); wall_hist_ = std::move(wall_hist); }
-  pair_out_ = std::move(pair_out);
+  if (!history_)
+    for (auto& ps : pair_state) ps.s = Vec3{};
+  pair_state_ = std::move(pair_state);
+  for (std::size_t q = 0; q < pair_f.size(); ++q) pair_rev_[pair_rev_slot_[q]].f = -pair_f[q];
+  if (history_) wall_hist_ = std::move(wall_hist);
   wall_out_ = std::move(wall_out);
   mesh_cand_ = std::move(mesh_cand);
   p_.x = x_now;

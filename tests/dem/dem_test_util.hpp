@@ -53,6 +53,7 @@ struct SimOptions {
   std::string tangential = "history";
   double skin = 0.0;
   int sort_every = 50;
+  bool near_list = true;
   double max_overlap_ratio = 0.5;
   dem::RestitutionInversion inversion = dem::RestitutionInversion::exact;
 };
@@ -64,6 +65,7 @@ inline std::unique_ptr<dem::Simulation> make_sim(const std::vector<dem::Material
   s.tangential = o.tangential;
   s.skin = o.skin;
   s.sort_every = o.sort_every;
+  s.near_list = o.near_list;
   s.max_overlap_ratio = o.max_overlap_ratio;
   dem::PairTable pt(mats, {}, o.inversion);
   return std::make_unique<dem::Simulation>(mats, pt, s);

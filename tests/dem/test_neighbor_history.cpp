@@ -258,6 +258,65 @@ TEST(SimulationHistory, SpringsSurviveRebuildsBitwiseAndResortingToRounding) {
   }
 }
 
+// Regression (was a bug in Simulation::rebuild): a contact that ends in the
+// very step of a rebuild must lose its tangential spring, as it does on any
+// other step. The rebuild used to restore the spring with the overlap reset,
+// so the force loop did not see the contact end and the next impact of the
+// same pair (or sphere and wall) started from the stale spring.
+TEST(SimulationHistory, ContactEndingAtARebuildLosesItsSpring) {
+  // Sphere B bounces (e = 0.5) on sphere A, which bounces on the floor: B
+  // falls with a sideways velocity and spin, so every impact loads a spring,
+  // and both contacts end and form again several times. A skin of 1e-3 R
+  // rebuilds the lists every few steps and keeps a pair that just separated
+  // in the list, so some contacts end at rebuild steps (a much smaller skin
+  // drops the pair from the list instead); a skin of 50 R never rebuilds.
+  // The runs must agree bit for bit.
+  // Without the near list (which also clears springs of pairs it leaves out,
+  // hiding the bug in most steps), and with it.
+  const double R = 1e-3;
+  auto run = [&](double skin, bool near_list, std::vector<int>& pair_contacts) {
+    SimOptions o;
+    o.dt = 2e-6;
+    o.gravity = {0, 0, -9.81};
+    o.skin = skin;
+    o.sort_every = 0;
+    o.near_list = near_list;
+    o.inversion = kPade;
+    auto sim = make_sim({material(0.5, 0.05, 0.4)}, o);
+    add_sphere(*sim, {0.4 * R, 0, 3.2 * R}, {0.05, 0.02, -0.1}, R, 0, {0, 30.0, 10.0});
+    add_sphere(*sim, {0, 0, 1.05 * R}, {0, 0, 0}, R, 1);
+    sim->walls().push_back(wall({0, 0, 0}, {0, 0, 1}, "floor"));
+    sim->setup();
+    for (long k = 0; k < 20000; ++k) {
+      sim->step();
+      pair_contacts.push_back(static_cast<int>(sim->contacts().size()));
+    }
+    return sim;
+  };
+  std::vector<int> ca, cb, cc;
+  auto a = run(1e-3 * R, false, ca);
+  auto b = run(50.0 * R, false, cb);
+  auto c = run(1e-3 * R, true, cc);
+  int pair_impacts = 0;
+  for (std::size_t k = 1; k < ca.size(); ++k) pair_impacts += ca[k] > 0 && ca[k - 1] == 0;
+  std::printf("[info] %d B-A impacts; %ld vs %ld rebuilds\n", pair_impacts, long(a->rebuild_count()),
+              long(b->rebuild_count()));
+  EXPECT_GE(pair_impacts, 2);  // the pair contact ended and formed again
+  EXPECT_GT(a->rebuild_count(), 1000);
+  EXPECT_EQ(b->rebuild_count(), 1);
+  EXPECT_EQ(ca, cb);
+  EXPECT_EQ(cc, cb);
+  const Snapshot sa = by_id(*a), sb = by_id(*b), sc = by_id(*c);
+  for (int id = 0; id < 2; ++id) {
+    EXPECT_TRUE(bitwise_equal(sa.x[id], sb.x[id]) && bitwise_equal(sa.v[id], sb.v[id]) &&
+                bitwise_equal(sa.w[id], sb.w[id]))
+        << "sphere " << id << " differs: dx = " << dem::norm(sa.x[id] - sb.x[id]) << " m";
+    EXPECT_TRUE(bitwise_equal(sc.x[id], sb.x[id]) && bitwise_equal(sc.v[id], sb.v[id]) &&
+                bitwise_equal(sc.w[id], sb.w[id]))
+        << "with the near list, sphere " << id << " differs: dx = " << dem::norm(sc.x[id] - sb.x[id]) << " m";
+  }
+}
+
 // Regression (was a bug in Simulation::rebuild): the wall-contact history
 // must survive rebuilds also when the neighbor list holds no sphere pair.
 TEST(SimulationHistory, WallHistorySurvivesRebuildWithoutPairs) {

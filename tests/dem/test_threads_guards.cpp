@@ -32,13 +32,14 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new SingleThreadByD
 
 // 400 polydisperse frictional spheres (r in [0.3, 1] mm) released with
 // random velocities into a 12 mm box under gravity.
-std::unique_ptr<dem::Simulation> box_of_spheres(int sort_every) {
+std::unique_ptr<dem::Simulation> box_of_spheres(int sort_every, bool near_list = true) {
   const double L = 12e-3;
   const dem::Material mat = material(0.5, 0.05, 0.4);
   SimOptions o;
   o.dt = ref_contact_time(0.5 * sphere_mass(mat, 0.3e-3), 0.15e-3, y_star_same(mat), 1.0) / 30.0;
   o.gravity = {0, 0, -9.81};
   o.sort_every = sort_every;
+  o.near_list = near_list;
   o.inversion = kPade;
   o.max_overlap_ratio = 0.1;
   auto sim = make_sim({mat}, o);
@@ -84,6 +85,37 @@ TEST(Threads, OneAndTwoThreadsGiveBitwiseEqualResults) {
   }
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(a->kinetic_energy(), b->kinetic_energy());
+  EXPECT_EQ(a->rebuild_count(), b->rebuild_count());
+}
+
+// The near list only leaves out pairs that are apart, so the run must be
+// bitwise the same as one that visits every pair of the neighbor list, through
+// contacts that form and end, near-list expiries and full rebuilds.
+TEST(NearList, GivesBitwiseTheSameRunAsVisitingEveryPair) {
+  auto a = box_of_spheres(10, true);
+  auto b = box_of_spheres(10, false);
+  std::size_t min_near = a->neighbors().size(), max_contacts = 0;
+  for (int k = 0; k < 40; ++k) {
+    a->run(50);
+    b->run(50);
+    min_near = std::min(min_near, a->near_size());
+    max_contacts = std::max(max_contacts, a->contact_count());
+  }
+  ASSERT_GT(a->rebuild_count(), 3);
+  ASSERT_GT(a->near_build_count(), a->rebuild_count());  // near lists also ran out between rebuilds
+  ASSERT_LT(min_near, a->neighbors().size());            // and left pairs out
+  ASSERT_EQ(b->near_size(), b->neighbors().size());      // b visited every pair
+  ASSERT_GT(max_contacts, 3u);
+  const auto& pa = a->particles();
+  const auto& pb = b->particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    for (int d = 0; d < 3; ++d)
+      differ += pa.id[i] != pb.id[i] || pa.x[i][d] != pb.x[i][d] || pa.v[i][d] != pb.v[i][d] ||
+                pa.omega[i][d] != pb.omega[i][d] || pa.f[i][d] != pb.f[i][d];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a->contact_count(), b->contact_count());
   EXPECT_EQ(a->rebuild_count(), b->rebuild_count());
 }
 
