@@ -405,6 +405,7 @@ void Simulation::gather_and_kick(bool kick) {
   const int n = static_cast<int>(p_.size());
   const Vec3 g = settings_.gravity;
   const int* rev_start = nl_.rev_start.data();
+  const int* rev_end = near_rev_end_.data();  // the near entries' shares only
   const PairReverse* rev = pair_rev_.data();
   const int* mstart = mesh_start_.data();
   const MeshOut* mout = mesh_out_.data();
@@ -420,7 +421,7 @@ void Simulation::gather_and_kick(bool kick) {
 #pragma omp parallel for schedule(static) reduction(|| : bad)
   for (int i = 0; i < n; ++i) {
     Vec3 f = f_out[i] + mass[i] * g, t = t_out[i];
-    for (int q = rev_start[i]; q < rev_start[i + 1]; ++q) {
+    for (int q = rev_start[i]; q < rev_end[i]; ++q) {
       f += rev[q].f;
       if constexpr (Tangential::history_size > 0) t += rev[q].t;
     }
@@ -465,7 +466,6 @@ void Simulation::rebuild() {
   pair_state_.assign(np, PairState{});
   pair_rev_.assign(np, PairReverse{});
   pair_rev_slot_.resize(np);
-  for (std::size_t q = 0; q < np; ++q) pair_rev_slot_[nl_.rev_pair[q]] = static_cast<int>(q);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     for (int q = nl_.start[i]; q < nl_.start[i + 1]; ++q) {
@@ -543,6 +543,8 @@ void Simulation::build_near(bool expired) {
   const int n = static_cast<int>(p_.size());
   near_.resize(nl_.other.size());
   near_end_.resize(n);
+  near_rev_end_.resize(n);
+  near_keep_.resize(nl_.other.size());
   const Vec3* x = p_.x.data();
   const double* r = p_.radius.data();
   const double ns = near_skin_;
@@ -552,15 +554,28 @@ void Simulation::build_near(bool expired) {
     for (int p = nl_.start[i]; p < nl_.start[i + 1]; ++p) {
       const int j = nl_.other[p];
       const double reach = r[i] + r[j] + ns;
-      if (norm2(x[j] - x[i]) < reach * reach) {
-        near_[e++] = NearEntry{p, j};
-      } else if (pair_state_[p].xi != 0.0 || norm2(pair_state_[p].s) > 0.0) {
-        // Apart and left out until the next build: clear what it kept now.
-        pair_state_[p] = PairState{};
-        pair_rev_[pair_rev_slot_[p]] = PairReverse{};
-      }
+      const bool keep = norm2(x[j] - x[i]) < reach * reach;
+      near_keep_[p] = keep;
+      if (keep) near_[e++] = NearEntry{p, j};
+      else pair_state_[p] = PairState{};  // apart and left out until the next build
     }
     near_end_[i] = e;
+  }
+  // The reverse shares of the near entries only, packed at the start of each
+  // sphere's reverse range in the reverse list's order (so the gather sums
+  // them in the same order as over the whole list); a left-out entry has no
+  // slot (-1). All shares are cleared: the force loop rewrites every touching one.
+  const int* rs = nl_.rev_start.data();
+  const int* rp = nl_.rev_pair.data();
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < n; ++j) {
+    int k = rs[j];
+    for (int q = rs[j]; q < rs[j + 1]; ++q) {
+      const int p = rp[q];
+      pair_rev_slot_[p] = near_keep_[p] ? k++ : -1;
+      pair_rev_[q] = PairReverse{};
+    }
+    near_rev_end_[j] = k;
   }
   x_at_near_ = p_.x;
   near_step_ = step_;
@@ -868,7 +883,8 @@ std::size_t Simulation::memory_bytes() const {
   b += (nl_.start.capacity() + nl_.other.capacity() + nl_.rev_start.capacity() + nl_.rev_pair.capacity()) * sizeof(int);
   b += pair_coef_.capacity() * sizeof(ContactCoefficients) + pair_state_.capacity() * sizeof(PairState) +
        pair_rev_.capacity() * sizeof(PairReverse) + near_.capacity() * sizeof(NearEntry) +
-       near_end_.capacity() * sizeof(int) + x_at_near_.capacity() * sizeof(Vec3) +
+       (near_end_.capacity() + near_rev_end_.capacity()) * sizeof(int) + near_keep_.capacity() +
+       x_at_near_.capacity() * sizeof(Vec3) +
        pair_rev_slot_.capacity() * sizeof(int);
   b += wall_coef_.capacity() * sizeof(ContactCoefficients) + wall_hist_.capacity() * sizeof(Vec3) +
        wall_out_.capacity() * sizeof(PairForce) + (wall_start_.capacity() + wall_id_.capacity()) * sizeof(int);

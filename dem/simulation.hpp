@@ -218,6 +218,8 @@ class Simulation {
   struct NearEntry { int p, j; };
   std::vector<NearEntry> near_;
   std::vector<int> near_end_;
+  std::vector<int> near_rev_end_;       // per sphere: end of its near reverse shares
+  std::vector<std::uint8_t> near_keep_;  // per entry: in the near list
   std::vector<Vec3> x_at_near_;
   double near_skin_ = 0.0;
   std::int64_t near_step_ = 0;  // the step it was built at

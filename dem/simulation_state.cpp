@@ -122,7 +122,8 @@ void Simulation::save_state(std::ostream& o) const {
   // v3: the pair records (history, overlap) and each pair's force on its home
   // sphere (for the contact output of a resumed run; the next step recomputes it).
   std::vector<Vec3> pair_f(pair_state_.size());
-  for (std::size_t q = 0; q < pair_f.size(); ++q) pair_f[q] = -pair_rev_[pair_rev_slot_[q]].f;
+  for (std::size_t q = 0; q < pair_f.size(); ++q)
+    if (pair_rev_slot_[q] >= 0) pair_f[q] = -pair_rev_[pair_rev_slot_[q]].f;  // else apart: no force
   put_vec(o, pair_state_); put_vec(o, pair_f);
   put_vec(o, wall_id_); put_vec(o, wall_hist_); put_vec(o, wall_out_);
   put_vec(o, mesh_cand_);
@@ -189,7 +190,6 @@ void Simulation::load_state(std::istream& in) {
   if (!history_)
     for (auto& ps : pair_state) ps.s = Vec3{};
   pair_state_ = std::move(pair_state);
-  for (std::size_t q = 0; q < pair_f.size(); ++q) pair_rev_[pair_rev_slot_[q]].f = -pair_f[q];
   if (history_) wall_hist_ = std::move(wall_hist);
   wall_out_ = std::move(wall_out);
   mesh_cand_ = std::move(mesh_cand);
@@ -199,6 +199,11 @@ void Simulation::load_state(std::istream& in) {
   rebuilds_ = rebuilds;
   moved_ = moved;
   for (auto& m : meshes_) m.wall.set_time(time_);
+  // The near list at the saved positions (every touching pair is in it), and
+  // the pair forces for the contact output until the next step rewrites them.
+  build_near(false);
+  for (std::size_t q = 0; q < pair_f.size(); ++q)
+    if (pair_rev_slot_[q] >= 0) pair_rev_[pair_rev_slot_[q]].f = -pair_f[q];
 }
 
 }  // namespace dem
