@@ -204,6 +204,91 @@ TEST(SpreadingQuick, SettleThenSpreadFromTheCheckpointEqualsAll) {
             std::string::npos);
 }
 
+// The quick case with heat: the supply platform held at 400 K, the powder
+// released at 300 K, every other wall adiabatic; through the settle, the
+// spread, and a resume from settled.bin. Checks: the energy that entered
+// through the platform is what the bodies store, and no body leaves
+// [300 K, 400 K] (maximum principle). The wall's energy is summed by the
+// trapezoid rule over each coupling interval (coupling/thermal_coupling.cpp)
+// while the powder lands on the hot platform, so the balance holds to that
+// rule's error (measured 0.3-0.6 %), asserted within 1 %.
+const char* kQuickHeat = R"(
+[thermal]
+initial_temperature = 300.0
+[[thermal.materials]]
+name = "ti64"
+conductivity = 7.0
+heat_capacity = 560.0
+[[thermal.walls]]
+name = "platform"
+temperature = 400.0
+conductivity = 7.0
+)";
+
+QuickRun run_quick_heat(const std::string& name, const std::vector<std::string>& sets = {}) {
+  std::ifstream in(kQuick);
+  std::stringstream ss;
+  ss << in.rdbuf() << kQuickHeat;
+  const cases::SpreadingCase sc = cases::parse_spreading_case(ss.str(), kQuick.parent_path(), sets);
+  cases::RunOptions opt;
+  opt.out_dir = temp_dir(name);
+  opt.threads = 1;
+  opt.quiet = true;
+  return {cases::run_spreading_case(sc, opt), *opt.out_dir};
+}
+
+TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesTheMechanicsExactly) {
+  const auto all = run_quick_heat("heat_all");
+  ASSERT_EQ(all.summary["status"], "completed");
+  ASSERT_TRUE(all.summary.contains("thermal"));
+  ASSERT_TRUE(all.summary.contains("spreading"));
+  const auto& th = all.summary["thermal"];
+  const double in = th["energy_in"].get<double>() - th["energy_out"].get<double>();
+  std::printf("[info] heat in %.4e J, stored %.4e J, residual %.3e J; T %.3f..%.3f K\n", in,
+              th["energy_stored"].get<double>(), th["balance_residual"].get<double>(), th["T_min"].get<double>(),
+              th["T_max"].get<double>());
+  EXPECT_GT(in, 0.0);
+  EXPECT_LT(std::abs(th["balance_residual"].get<double>()), 1e-2 * in);
+  EXPECT_GT(th["T_max"].get<double>(), 300.1);  // the platform heated the powder on it
+  EXPECT_LE(th["T_max"].get<double>(), 400.0 + 1e-6);
+  EXPECT_GE(th["T_min"].get<double>(), 300.0 - 1e-6);
+  EXPECT_TRUE(fs::exists(all.dir / "thermal.csv"));
+  // Settle, then spread from settled.bin: the same run, heat included.
+  const auto settle = run_quick_heat("heat_settle", {"spreading.phase=\"settle\""});
+  ASSERT_EQ(settle.summary["status"], "completed");
+  const std::string bin = (settle.dir / "settled.bin").string();
+  const auto spread =
+      run_quick_heat("heat_spread", {"spreading.phase=\"spread\"", "spreading.initial_state=\"" + bin + "\""});
+  ASSERT_EQ(spread.summary["status"], "completed");
+  // The mechanics continue bit for bit. The heat does not (known, see
+  // docs/thermal.md "The settle/spread split with heat"): the uninterrupted
+  // run takes settled.bin at the first coupling-interval end after the settle
+  // time and keeps its interval grid, the resumed run starts a new grid
+  // there, and with the powder landing on the hot platform the coupling's
+  // splitting error is kelvins. The difference is printed, not asserted.
+  const auto rows = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::string line;
+    std::vector<std::pair<std::string, double>> out;  // (every column but T, T)
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const auto k = line.rfind(',');
+      out.push_back({line.substr(0, k), std::stod(line.substr(k + 1))});
+    }
+    return out;
+  };
+  const auto ra = rows(all.dir / "final.csv"), rb = rows(spread.dir / "final.csv");
+  ASSERT_EQ(ra.size(), rb.size());
+  ASSERT_GT(ra.size(), 300u);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra[k].first, rb[k].first) << "row " << k;
+    worst = std::max(worst, std::abs(ra[k].second - rb[k].second));
+  }
+  std::printf("[info] resumed vs uninterrupted: largest temperature difference %.3e K\n", worst);
+  for (const auto* r : {&all, &settle, &spread}) fs::remove_all(r->dir);
+}
+
 TEST(SpreadingCaseFile, SpreadFromTheCheckpointRefusesChangedSettleKeys) {
   // A short settle (1.1 ms to the rake start) gives a settled.bin to check against.
   const std::string short_settle = "spreading.settle_time=1e-4";
