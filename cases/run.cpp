@@ -297,7 +297,7 @@ nlohmann::json run_case(const Case& c, const RunOptions& opt) {
             }
             maybe_snapshot();
           },
-          c.output.frame_interval);
+          c.output.frame_interval, snap_due ? *opt.snapshot_time : INFINITY);
     } else
     for (std::int64_t s = sim.step_count(); s < steps; ++s) {
       sim.step();

@@ -33,8 +33,9 @@ struct RunOptions {
   bool fresh_outputs = false;
   // A full checkpoint at one moment (spreading: settled.bin when the rake
   // starts): at the end of the first step whose time is at or after
-  // snapshot_time - dt/2, after that step's outputs (with [thermal]: at the
-  // first interval end from then on), only if the run starts before it.
+  // snapshot_time - dt/2, after that step's outputs (with [thermal]: a coupling
+  // interval ends there, and the snapshot is taken at that interval end), only
+  // if the run starts before it.
   // snapshot_keys are recorded in it; on_snapshot runs just before it is written.
   std::optional<double> snapshot_time;
   std::filesystem::path snapshot_file;

@@ -269,7 +269,7 @@ void ThermalCoupling::advance_frozen(double t1) {
 }
 
 void ThermalCoupling::run(const std::function<void()>& after_step, const std::function<void()>& after_interval,
-                          double sync) {
+                          double sync, double break_at) {
   for (; phase_ < spec_.phases.size(); ++phase_, phase_started_ = false) {
     const Phase& phase = spec_.phases[phase_];
     if (!phase_started_) {
@@ -291,6 +291,8 @@ void ThermalCoupling::run(const std::function<void()>& after_step, const std::fu
           const double next = (std::floor(t_ / sync + 1e-9) + 1.0) * sync;
           k = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((next - t_) / dt - 1e-6)), 1, k);
         }
+        if (std::isfinite(break_at) && break_at - t_ > 0.5 * dt)  // and at the first step at or after break_at - dt/2
+          k = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil((break_at - t_) / dt - 0.5)), 1, k);
         advance_dem(k, after_step);
         phase_steps_done_ += k;
         if (after_interval) after_interval();
@@ -305,6 +307,7 @@ void ThermalCoupling::run(const std::function<void()>& after_step, const std::fu
         if (next - t_ <= eps) next += sync;
         t1 = std::min(t1, next);
       }
+      if (std::isfinite(break_at) && break_at - t_ > eps) t1 = std::min(t1, break_at);
       if (t_end - t1 <= eps) t1 = t_end;
       advance_frozen(t1);
       if (after_interval) after_interval();

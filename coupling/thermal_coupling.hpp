@@ -36,6 +36,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <iosfwd>
 #include <memory>
 #include <vector>
@@ -65,9 +66,10 @@ class ThermalCoupling {
   /// Runs the phases, from where the last call (or the state restored by load_state) stopped: a second
   /// call after all phases returns at once. after_step runs after each DEM step, after_interval after
   /// each interval. Intervals also end at the multiples of sync_interval (s, 0: none), for outputs (a DEM
-  /// phase at the first step at or after it).
+  /// phase at the first step at or after it), and at break_at (s): a run that stops there and one
+  /// that goes on then share their intervals, so a checkpoint taken there resumes exactly.
   void run(const std::function<void()>& after_step, const std::function<void()>& after_interval,
-           double sync_interval = 0.0);
+           double sync_interval = 0.0, double break_at = std::numeric_limits<double>::infinity());
   /// One interval of a DEM phase: `steps` DEM steps, then heat over them (steps 1-4 above).
   void advance_dem(std::int64_t steps, const std::function<void()>& after_step = {});
   /// Heat only, on the frozen bed, from time() to t1.

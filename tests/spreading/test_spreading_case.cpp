@@ -207,8 +207,8 @@ TEST(SpreadingQuick, SettleThenSpreadFromTheCheckpointEqualsAll) {
 // The quick case with heat: the supply platform held at 400 K, the powder
 // released at 300 K, every other wall adiabatic; through the settle, the
 // spread, and a resume from settled.bin. Checks: the energy that entered
-// through the platform is what the bodies store, and no body leaves
-// [300 K, 400 K] (maximum principle). The wall's energy is summed by the
+// through the platform is what the bodies store, no body leaves
+// [300 K, 400 K] (maximum principle), and the resumed run is the same run. The wall's energy is summed by the
 // trapezoid rule over each coupling interval (coupling/thermal_coupling.cpp)
 // while the powder lands on the hot platform, so the balance holds to that
 // rule's error (measured 0.3-0.6 %), asserted within 1 %.
@@ -237,7 +237,7 @@ QuickRun run_quick_heat(const std::string& name, const std::vector<std::string>&
   return {cases::run_spreading_case(sc, opt), *opt.out_dir};
 }
 
-TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesTheMechanicsExactly) {
+TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesExactly) {
   const auto all = run_quick_heat("heat_all");
   ASSERT_EQ(all.summary["status"], "completed");
   ASSERT_TRUE(all.summary.contains("thermal"));
@@ -260,32 +260,12 @@ TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesTheMechanicsExactly) 
   const auto spread =
       run_quick_heat("heat_spread", {"spreading.phase=\"spread\"", "spreading.initial_state=\"" + bin + "\""});
   ASSERT_EQ(spread.summary["status"], "completed");
-  // The mechanics continue bit for bit. The heat does not (known, see
-  // docs/thermal.md "The settle/spread split with heat"): the uninterrupted
-  // run takes settled.bin at the first coupling-interval end after the settle
-  // time and keeps its interval grid, the resumed run starts a new grid
-  // there, and with the powder landing on the hot platform the coupling's
-  // splitting error is kelvins. The difference is printed, not asserted.
-  const auto rows = [](const fs::path& f) {
-    std::ifstream in(f);
-    std::string line;
-    std::vector<std::pair<std::string, double>> out;  // (every column but T, T)
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      const auto k = line.rfind(',');
-      out.push_back({line.substr(0, k), std::stod(line.substr(k + 1))});
-    }
-    return out;
-  };
-  const auto ra = rows(all.dir / "final.csv"), rb = rows(spread.dir / "final.csv");
-  ASSERT_EQ(ra.size(), rb.size());
-  ASSERT_GT(ra.size(), 300u);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < ra.size(); ++k) {
-    EXPECT_EQ(ra[k].first, rb[k].first) << "row " << k;
-    worst = std::max(worst, std::abs(ra[k].second - rb[k].second));
-  }
-  std::printf("[info] resumed vs uninterrupted: largest temperature difference %.3e K\n", worst);
+  // The spread run continues the settle run bit for bit, temperatures included: the
+  // uninterrupted run ends a coupling interval at the settle time too, so both integrate
+  // the heat over the same intervals (before that fix, some bodies differed by 6.6 K).
+  EXPECT_EQ(slurp(all.dir / "final.csv"), slurp(spread.dir / "final.csv"));
+  EXPECT_EQ(spread.summary["thermal"]["T_max"], th["T_max"]);
+  EXPECT_EQ(spread.summary["thermal"]["energy_stored"], th["energy_stored"]);
   for (const auto* r : {&all, &settle, &spread}) fs::remove_all(r->dir);
 }
 
