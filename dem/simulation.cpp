@@ -292,10 +292,11 @@ void Simulation::compute_forces() {
       }
       f_home[i] = fi;
       t_home[i] = ti;
-      // Branch-free staging: every entry is written at slot m and kept (m
-      // advances) only when touching; about half the entries touch, so a
-      // branch on it would be mispredicted half the time (measured: staging
-      // only the geometry and gathering the rest for the kept entries is slower).
+      // Branch-free staging of the near list: every entry is written at slot m
+      // and kept (m advances) only when touching; a quarter of the near entries
+      // do not touch (half of the whole list's), unpredictably, so a branch on it
+      // would be mispredicted often (measured on the whole list: staging only the
+      // geometry and gathering the rest for the kept entries is slower).
       for (int e = start[i]; e < near_end[i]; ++e) {
         const int p = near[e].p, j = near[e].j;
         const Vec3 d = x[j] - xi_;

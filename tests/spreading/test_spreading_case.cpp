@@ -31,8 +31,19 @@ struct QuickRun {
   fs::path dir;
 };
 
-QuickRun run_quick(const std::string& name, const std::vector<std::string>& sets = {}) {
-  const cases::SpreadingCase sc = cases::load_spreading_case(kQuick, sets);
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The quick case, with `extra` (TOML tables) appended to its file when given.
+QuickRun run_quick(const std::string& name, const std::vector<std::string>& sets = {},
+                   const std::string& extra = {}) {
+  const cases::SpreadingCase sc = extra.empty()
+                                      ? cases::load_spreading_case(kQuick, sets)
+                                      : cases::parse_spreading_case(slurp(kQuick) + extra, kQuick.parent_path(), sets);
   cases::RunOptions opt;
   opt.out_dir = temp_dir(name);
   opt.threads = 1;
@@ -150,13 +161,6 @@ TEST(SpreadingQuick, SpreadFromTheSettledState) {
   EXPECT_EQ(static_cast<int>(scene.sim->bodies().count() + std::count(p.body.begin(), p.body.end(), -1)), 160);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(SpreadingQuick, SettleThenSpreadFromTheCheckpointEqualsAll) {
   // Phase "settle", then phase "spread" from its settled.bin, is phase "all" bit for bit.
   const auto settle = run_quick("settle", {"spreading.phase=\"settle\""});
@@ -225,20 +229,8 @@ temperature = 400.0
 conductivity = 7.0
 )";
 
-QuickRun run_quick_heat(const std::string& name, const std::vector<std::string>& sets = {}) {
-  std::ifstream in(kQuick);
-  std::stringstream ss;
-  ss << in.rdbuf() << kQuickHeat;
-  const cases::SpreadingCase sc = cases::parse_spreading_case(ss.str(), kQuick.parent_path(), sets);
-  cases::RunOptions opt;
-  opt.out_dir = temp_dir(name);
-  opt.threads = 1;
-  opt.quiet = true;
-  return {cases::run_spreading_case(sc, opt), *opt.out_dir};
-}
-
 TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesExactly) {
-  const auto all = run_quick_heat("heat_all");
+  const auto all = run_quick("heat_all", {}, kQuickHeat);
   ASSERT_EQ(all.summary["status"], "completed");
   ASSERT_TRUE(all.summary.contains("thermal"));
   ASSERT_TRUE(all.summary.contains("spreading"));
@@ -254,11 +246,11 @@ TEST(SpreadingQuickHeat, HeatIsConservedAndTheSpreadResumesExactly) {
   EXPECT_GE(th["T_min"].get<double>(), 300.0 - 1e-6);
   EXPECT_TRUE(fs::exists(all.dir / "thermal.csv"));
   // Settle, then spread from settled.bin: the same run, heat included.
-  const auto settle = run_quick_heat("heat_settle", {"spreading.phase=\"settle\""});
+  const auto settle = run_quick("heat_settle", {"spreading.phase=\"settle\""}, kQuickHeat);
   ASSERT_EQ(settle.summary["status"], "completed");
   const std::string bin = (settle.dir / "settled.bin").string();
   const auto spread =
-      run_quick_heat("heat_spread", {"spreading.phase=\"spread\"", "spreading.initial_state=\"" + bin + "\""});
+      run_quick("heat_spread", {"spreading.phase=\"spread\"", "spreading.initial_state=\"" + bin + "\""}, kQuickHeat);
   ASSERT_EQ(spread.summary["status"], "completed");
   // The spread run continues the settle run bit for bit, temperatures included: the
   // uninterrupted run ends a coupling interval at the settle time too, so both integrate
